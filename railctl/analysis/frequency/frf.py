@@ -22,7 +22,7 @@ from __future__ import annotations
 import control
 import numpy as np
 
-from railctl.analysis.frequency.kernel import ss_frf, ss_frf_weighted
+from railctl.analysis.frequency.kernel import delay_weights, ss_frf, ss_frf_delayed
 from railctl.analysis.modal.modes import modes
 from railctl.analysis.system import as_track_system, signal_view
 from railctl.config import public_entry
@@ -38,6 +38,7 @@ from railctl.errors import (
 
 __all__ = [
     "channel_weights",
+    "track_channels",
     "combine_wheelsets",
     "frf",
     "frf_matrix",
@@ -139,6 +140,25 @@ def channel_weights(omega, distances, speed, n_wheelsets) -> np.ndarray:
         ``exp(-i w a_i / v) * (1, i w, (i w)^2)``.
     """
     w = np.asarray(omega, dtype=float).reshape(-1)
+    return delay_weights(*track_channels(distances, speed, n_wheelsets), w).T
+
+
+def track_channels(distances, speed, n_wheelsets):
+    """Delay and derivative order of each track input channel (Eq. 5-2a-c).
+
+    Parameters
+    ----------
+    distances, speed, n_wheelsets
+        As for :func:`channel_weights`.
+
+    Returns
+    -------
+    delays : ndarray, shape (3 n_wheelsets,)
+        ``a_i / v`` of the channel's wheelset. [s]
+    powers : ndarray of int, shape (3 n_wheelsets,)
+        0, 1, 2 for ``zt_i``, ``zt_i_dot``, ``zt_i_ddot``; input order as
+        :func:`channel_weights`.
+    """
     a = np.asarray(distances, dtype=float).reshape(-1)
     if a.size != n_wheelsets:
         raise ParameterError(
@@ -146,16 +166,10 @@ def channel_weights(omega, distances, speed, n_wheelsets) -> np.ndarray:
         )
     if speed is None and np.any(a != 0):
         raise ParameterError("speed", None, "is required (> 0, m/s) when the wheelsets are apart")
-    out = np.empty((3 * n_wheelsets, w.size), dtype=complex)  # frequencies last, transposed below
-    delay = out[0 : 2 * n_wheelsets : 2]
-    delay[:] = 1.0
-    if speed is not None:
-        apart = np.flatnonzero(a != 0)
-        phase = (a[apart, None] / check_positive("speed", speed)) * w[None, :]
-        delay[apart] = np.cos(phase) - 1j * np.sin(phase)
-    out[1 : 2 * n_wheelsets : 2] = delay * (1j * w)
-    out[2 * n_wheelsets :] = delay * (-w * w)
-    return out.T
+    tau = a / check_positive("speed", speed) if speed is not None else a
+    delays = np.concatenate([np.repeat(tau, 2), tau])
+    powers = np.concatenate([np.tile([0, 1], n_wheelsets), np.full(n_wheelsets, 2)])
+    return delays, powers
 
 
 def combine_wheelsets(H_raw, omega, distances, speed, n_wheelsets) -> np.ndarray:
@@ -329,13 +343,13 @@ def frf(
         H = combine_wheelsets(_raw_control(vehicle, rows, cols, w), w, *args)
     else:
         A, B, C, D = vehicle.abcd()
-        H = ss_frf_weighted(
+        H = ss_frf_delayed(
             A,
             B[:, cols],
             C[rows],
             D[np.ix_(rows, cols)],
             w,
-            channel_weights(w, *args),
+            *track_channels(*args),
             method="auto" if method == "fast" else method,
         )
     H = _finite(H, w).T[inverse]  # (n_names, n_freq)

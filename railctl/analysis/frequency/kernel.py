@@ -41,9 +41,13 @@ import scipy.linalg
 from railctl.config import public_entry
 from railctl.errors import ParameterError, check_choice
 
+from .pairs import numerators, pair_sum, real_modes
+
 __all__ = [
     "ss_frf",
     "ss_frf_weighted",
+    "ss_frf_delayed",
+    "delay_weights",
     "select_method",
     "modal_condition",
     "MODAL_COND_LIMIT",
@@ -62,7 +66,6 @@ KERNEL_METHODS = ("auto", "modal", "hessenberg")
 
 _SERIES_RATIO = 0.5  # |s| / |lambda| bound where the series are used (remainder ~ 0.5^3)
 _CHUNK_BYTES = 32 * 2**20  # working memory of one Hessenberg batch
-_PAIR_BLOCK = 8192  # modes x frequencies per block of the real-pair kernel (in cache)
 _BLAS_BLOCK = 65536  # OpenBLAS runs a complex GEMM single-threaded up to m*n*k = 65536
 
 
@@ -234,96 +237,76 @@ def _modal_group(modal, M, s, kind, c, Uw):
     return block
 
 
-def _real_pairs(lam, W, U):
-    """Real-form residues of a real system's modes, or None when ``lam`` is not
-    conjugate-closed (complex ``A``).
+def delay_weights(delays, powers, omega) -> np.ndarray:
+    """Weights ``exp(-i w delays_i) (i w)^powers_i`` of delayed derivative inputs.
 
-    The two terms of a conjugate pair ``lambda = a + i b`` (``b > 0``) with
-    residue ``R`` sum to ``(alpha s + beta) / (s^2 - 2 a s + |lambda|^2)``,
-    ``alpha = 2 Re R``, ``beta = -2 (a Re R + b Im R)``; a real mode keeps
-    ``R / (s - a)`` with a real ``R``. Returns ``(mag, a, coef, ar, Rr)``: ``coef``
-    stacks ``beta`` over ``alpha`` (2 E, k) for the E = n_out n_live entries.
+    Parameters
+    ----------
+    delays : ndarray, shape (n_in,)
+        Delay of each input. [s]
+    powers : ndarray of int, shape (n_in,)
+        Derivative order of each input.
+    omega : ndarray, shape (m,)
+        Circular frequencies. [rad/s]
+
+    Returns
+    -------
+    ndarray of complex, shape (n_in, m)
+        ``(i w)^k`` by repeated products, so ``(i w)^2 = -w^2`` exactly.
     """
-    up, real = np.flatnonzero(lam.imag > 0), np.flatnonzero(lam.imag == 0)
-    if 2 * up.size + real.size != lam.size or (up.size and up[-1] + 1 >= lam.size):
-        return None
-    if not np.array_equal(lam[up + 1], lam[up].conj()):
-        return None
-    E = W.shape[0] * U.shape[1]
-    R = (W[:, None, up] * U.T[None, :, up]).reshape(E, up.size)
-    a, b = lam[up].real, lam[up].imag
-    coef = np.concatenate([-2.0 * (a * R.real + b * R.imag), 2.0 * R.real])
-    Rr = (W[:, None, real] * U.T[None, :, real]).reshape(E, real.size).real
-    return np.abs(lam[up]), a, coef, lam[real].real, Rr
+    taus, which = np.unique(delays, return_inverse=True)
+    phase = taus[:, None] * omega  # trigonometry once per distinct delay
+    out = (np.cos(phase) - 1j * np.sin(phase))[which.reshape(-1)]
+    s_k = np.ones(omega.size, dtype=complex)
+    for k in range(1, int(powers.max(initial=0)) + 1):
+        s_k = s_k * (1j * omega)
+        out[powers == k] *= s_k
+    return out
 
 
-def _pair_group(pairs, w):
-    """Modal sum without ``D`` at real frequencies ``w`` from :func:`_real_pairs`, (E, m).
-
-    With ``P = |lambda|^2 - w^2``, ``Q = -2 a w``, ``N = P^2 + Q^2``, ``u = P / N``,
-    ``v = Q / N``: ``Re H = beta u + w alpha v``, ``Im H = w alpha u - beta v``; in
-    real arithmetic, half the modes, one product per block of frequencies (blocks
-    of ``_PAIR_BLOCK`` modes x frequencies keep the temporaries in cache).
-    """
-    mag, a, coef, ar, Rr = pairs
-    E = coef.shape[0] // 2
-    H, step = np.empty((E, w.size), dtype=complex), max(256, _PAIR_BLOCK // max(1, mag.size))
-    for start in range(0, w.size, step):
-        wb = w[start : start + step]
-        m = wb.size
-        P = (mag[:, None] - wb) * (mag[:, None] + wb)
-        Q = (-2.0 * a)[:, None] * wb
-        N = P * P + Q * Q
-        X = coef @ np.concatenate([P / N, Q / N], axis=1)
-        Hb = H[:, start : start + m]
-        Hb.real = X[:E, :m] + wb * X[E:, m:]
-        Hb.imag = wb * X[E:, :m] - X[:E, m:]
-        if ar.size:  # R / (i w - a) = -R (a + i w) / (a^2 + w^2)
-            g = 1.0 / (ar[:, None] ** 2 + wb * wb)
-            Hb.real -= (Rr * ar) @ g
-            Hb.imag -= wb * (Rr @ g)
-    return H
+def _track_weights(track, w):
+    return delay_weights(track[0], track[1], w)
 
 
-def _plain_pairs(pairs, D, live, w, c):
-    """Plain-region response from the real pairs: (n_out n_in, m) or weighted (n_out, m)."""
-    n_out, n_in = D.shape
-    Hp = _pair_group(pairs, w).reshape(n_out, live.size, w.size)
-    Dc = np.asarray(D, dtype=complex)
-    if c is None and live.size == n_in:
-        Hp += Dc[:, :, None]
-        return Hp.reshape(n_out * n_in, w.size)
-    if c is None:
-        out = np.broadcast_to(Dc[:, :, None], (n_out, n_in, w.size)).copy()
-        out[:, live] += Hp
-        return out.reshape(n_out * n_in, w.size)
-    out = np.einsum("oim,im->om", Hp, c[live])
-    return out + _mm(Dc, c) if np.any(D) else out
-
-
-def _modal_frf(Ab, Bb, Cb, D, s, weights=None, eig=None):
+def _modal_frf(Ab, Bb, Cb, D, s, weights=None, eig=None, track=None):
     """Modal kernel with direct series terms at both ends (see module docstring).
 
-    Frequencies in blocks of bounded memory. Without ``weights``: shape
-    (m, n_out, n_in). With ``weights`` of shape (n_in, m): the weighted sum over
-    the inputs, shape (m, n_out).
+    Frequencies in blocks of bounded memory. Without ``weights`` or ``track``:
+    shape (m, n_out, n_in). With ``weights`` of shape (n_in, m), or ``track =
+    (delays, powers)`` (weights ``exp(-i w delays_i) (i w)^powers_i``): the
+    weighted sum over the inputs, shape (m, n_out). For a real system the
+    plain region is summed in real form (:mod:`.pairs`), a track-weighted one
+    with the channels of equal delay combined into one numerator.
     """
     lam, V, _ = eig if eig is not None else _eig(Ab)
     n_out, n_in = Cb.shape[0], Bb.shape[1]
     live = np.flatnonzero(np.any(Bb != 0, axis=0))  # inputs that drive the states
     W, U = Cb @ V, np.linalg.solve(V, Bb[:, live])
+    weighted = weights is not None or track is not None
     PT = None
-    if weights is None:
+    if not weighted:
         PT = np.zeros((n_out, n_in, lam.size), dtype=complex)
         PT[:, live] = W[:, None, :] * U.T[None, :, :]  # residues
         PT = PT.reshape(n_out * n_in, lam.size)
     step = max(64, _CHUNK_BYTES // (16 * (lam.size + 2 * n_out * n_in)))  # bounded memory
     modal = (lam, W, U, PT, live)
     real = np.isrealobj(Ab) and np.isrealobj(Bb) and np.isrealobj(Cb)  # residue pairs conjugate
-    pairs = _real_pairs(lam, W, U) if real else None
-    H = np.empty((n_out * (1 if weights is not None else n_in), s.size), dtype=complex)
+    modes = real_modes(lam, W, U, n_in, live) if real else None
+    fused = None
+    if modes is not None and track is not None:
+        delays, group = np.unique(track[0], return_inverse=True)
+        fused = numerators(modes, D, track[1], group.reshape(-1)) + (delays,)
+    elif modes is not None:
+        fused = numerators(modes, D) + (None,)
+    H = np.empty((n_out * (1 if weighted else n_in), s.size), dtype=complex)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for idx, kind in _regions(lam, s.imag):
+            if kind == "plain" and fused is not None and weights is None:
+                if isinstance(idx, slice):  # written in place, no second copy
+                    pair_sum(modes, *fused[:3], s[idx].imag, fused[3], out=H[:, idx])
+                else:
+                    H[:, idx] = pair_sum(modes, *fused[:3], s[idx].imag, fused[3])
+                continue
             M = (
                 np.asarray(D, dtype=complex)[None]
                 if kind == "plain"
@@ -333,14 +316,16 @@ def _modal_frf(Ab, Bb, Cb, D, s, weights=None, eig=None):
             for a in range(0, pos.size, step):
                 sel = pos[a : a + step]
                 sel = sel if isinstance(idx, np.ndarray) else slice(sel[0], sel[-1] + 1)
-                c = None if weights is None else weights[:, sel]
-                if kind == "plain" and pairs is not None:
-                    H[:, sel] = _plain_pairs(pairs, D, live, s[sel].imag, c)
+                c = weights[:, sel] if weights is not None else None
+                c = _track_weights(track, s[sel].imag) if track is not None else c
+                if kind == "plain" and fused is not None:  # general weights, real form
+                    Hp = pair_sum(modes, *fused[:3], s[sel].imag)
+                    H[:, sel] = np.einsum("oim,im->om", Hp.reshape(n_out, n_in, -1), c)
                     continue
                 H[:, sel] = _modal_group(
                     modal, M, s[sel], kind, c, None if c is None else _mm(U, c[live])
                 )
-    shape = (n_out,) if weights is not None else (n_out, n_in)
+    shape = (n_out,) if weighted else (n_out, n_in)
     return np.moveaxis(H.reshape(shape + (s.size,)), -1, 0)
 
 
@@ -402,7 +387,20 @@ def _omega_array(omega) -> np.ndarray:
     return w
 
 
-def _kernel(A, B, C, D, omega, weights, method):
+def _check_track(delays, powers, n_in):
+    """``(delays, powers)`` as float and int arrays of one entry per input, or an error."""
+    d = np.asarray(delays, dtype=float).reshape(-1)
+    if d.size != n_in or not np.all(np.isfinite(d)):
+        raise ParameterError(
+            "delays", d.tolist(), f"must be {n_in} finite numbers [s] (one per input)"
+        )
+    k = np.asarray(powers).reshape(-1)
+    if k.size != n_in or k.dtype.kind not in "iu" or np.any(k < 0):
+        raise ParameterError("powers", k.tolist(), f"must be {n_in} integers >= 0 (one per input)")
+    return d, k.astype(int)
+
+
+def _kernel(A, B, C, D, omega, weights, method, track=None):
     check_choice("method", method, KERNEL_METHODS)
     A, B, C, D = _system_arrays(A, B, C, D)
     s = 1j * _omega_array(omega)
@@ -414,6 +412,10 @@ def _kernel(A, B, C, D, omega, weights, method):
                 weights.shape,
                 f"must be finite with shape (n_omega, n_in) = {(s.size, B.shape[1])}",
             )
+    if track is not None:
+        track = _check_track(*track, B.shape[1])
+    if A.shape[0] == 0 or method == "hessenberg":
+        weights = _track_weights(track, s.imag).T if track is not None else weights
     if A.shape[0] == 0:
         Dc = D.astype(complex)
         return (
@@ -426,8 +428,9 @@ def _kernel(A, B, C, D, omega, weights, method):
         return _hessenberg_frf(Ab, Bb, Cb, D, s, weights)
     eig = _eig(Ab)
     if method == "auto" and not (eig[2] <= MODAL_COND_LIMIT and np.all(np.isfinite(eig[0]))):
+        weights = _track_weights(track, s.imag).T if track is not None else weights
         return _hessenberg_frf(Ab, Bb, Cb, D, s, weights)
-    return _modal_frf(Ab, Bb, Cb, D, s, None if weights is None else weights.T, eig)
+    return _modal_frf(Ab, Bb, Cb, D, s, None if weights is None else weights.T, eig, track)
 
 
 @public_entry
@@ -478,6 +481,34 @@ def ss_frf_weighted(A, B, C, D, omega, weights, *, method="auto") -> np.ndarray:
     if weights is None:
         raise ParameterError("weights", None, "must be an array of shape (n_omega, n_in)")
     return _kernel(A, B, C, D, omega, weights, method)
+
+
+@public_entry
+def ss_frf_delayed(A, B, C, D, omega, delays, powers, *, method="auto") -> np.ndarray:
+    """Response to delayed inputs and their time derivatives: the track input (Eq. 5-2b,c).
+
+    ``Y[w, o] = sum_i H[w, o, i] exp(-i w delays[i]) (i w)^powers[i]`` with ``H``
+    of :func:`ss_frf`: input ``i`` carries the ``powers[i]``-th derivative of one
+    excitation, ``delays[i]`` later (for a wheelset ``a_i / v``). The same as
+    :func:`ss_frf_weighted` with those weights; the modal kernel of a real
+    system folds the derivative channels of equal delay into one
+    real-coefficient numerator per mode (:mod:`railctl.analysis.frequency.pairs`),
+    so a vehicle with ``N`` wheelsets costs ``N`` entries per output, not ``3 N``.
+
+    Parameters
+    ----------
+    A, B, C, D, omega, method
+        As for :func:`ss_frf`.
+    delays : array_like, shape (n_in,)
+        Delay of each input. [s]
+    powers : array_like of int, shape (n_in,)
+        Derivative order of each input (0 displacement, 1 velocity, 2 acceleration).
+
+    Returns
+    -------
+    ndarray of complex, shape (n_omega, n_out)
+    """
+    return _kernel(A, B, C, D, omega, None, method, (delays, powers))
 
 
 # --------------------------------------------------------------------------- vehicle level
