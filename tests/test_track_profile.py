@@ -50,6 +50,23 @@ def test_derivatives_equal_at_and_check_the_range():
         p.derivatives([1.0, 10.5])
 
 
+def test_channels_are_the_time_derivatives_at_speed():
+    # Eq. 5-2a-c: zt = z(s), zt_dot = v z'(s), zt_ddot = v^2 z''(s). Reference: the
+    # cubic's exact derivatives (the not-a-knot spline reproduces a cubic exactly, so
+    # 1e-12 relative covers rounding); the height column is bit-identical to at().
+    p, v = _cubic_profile(), 55.0
+    q = np.array([[0.0, 0.37, 5.5], [9.99, 10.0, 2.0]])
+    ch = p.channels(q, v)
+    assert ch.shape == (2, 3, 3)
+    np.testing.assert_array_equal(ch[..., 0], p.at(q))
+    np.testing.assert_allclose(ch[..., 1], v * 1e-3 * (3 * q**2 - 4 * q + 1), rtol=1e-12)
+    np.testing.assert_allclose(ch[..., 2], v * v * 1e-3 * (6 * q - 4), rtol=1e-12)
+    with pytest.raises(ParameterError, match="speed"):
+        p.channels(q, 0.0)
+    with pytest.raises(ParameterError, match=r"range \[0, 10\]"):
+        p.channels([1.0, 10.5], v)
+
+
 @pytest.mark.parametrize("q", [-0.1, 10.5, [1.0, 11.0]])
 def test_query_outside_range(q):
     with pytest.raises(ParameterError, match=r"range \[0, 10\]"):

@@ -19,9 +19,9 @@ import warnings
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import CubicSpline
+from scipy.interpolate import CubicSpline, PPoly
 
-from railctl.errors import ParameterError
+from railctl.errors import ParameterError, check_positive
 from railctl.track.units import UnitWarning, check_str_choice
 
 __all__ = [
@@ -99,7 +99,7 @@ class Profile:
     exactly. It is built on first use and cached.
     """
 
-    __slots__ = ("_s", "_z", "_name", "_spline")
+    __slots__ = ("_s", "_z", "_name", "_spline", "_stack")
 
     def __init__(self, s, z, name: str = ""):
         s_arr = _checked_samples("s", s)
@@ -123,6 +123,7 @@ class Profile:
         object.__setattr__(self, "_z", z_arr)
         object.__setattr__(self, "_name", str(name))
         object.__setattr__(self, "_spline", None)
+        object.__setattr__(self, "_stack", None)
 
     def __setattr__(self, key, value):
         raise AttributeError(f"Profile is immutable; cannot set {key!r}")
@@ -183,6 +184,19 @@ class Profile:
             object.__setattr__(self, "_spline", CubicSpline(self._s, self._z))
         return self._spline
 
+    def _get_stack(self) -> PPoly:
+        """The spline and its first two derivatives as one piecewise polynomial with
+        three values per point: one interval search gives all three (``PPoly``
+        evaluates trailing dimensions together). Built on first use, cached."""
+        if self._stack is None:
+            spline = self._get_spline()
+            c = np.zeros(spline.c.shape + (3,))
+            c[..., 0] = spline.c
+            c[1:, :, 1] = spline.derivative(1).c  # degree 2, leading zero row
+            c[2:, :, 2] = spline.derivative(2).c  # degree 1
+            object.__setattr__(self, "_stack", PPoly(c, spline.x))
+        return self._stack
+
     def at(self, s_query, derivative: int = 0):
         """Interpolated height, slope or curvature at arbitrary positions.
 
@@ -216,7 +230,9 @@ class Profile:
             or derivative not in (0, 1, 2)
         ):
             raise ParameterError("derivative", derivative, "must be one of 0, 1, 2 (an integer)")
-        out = self._get_spline()(self._inside(s_query), nu=derivative)
+        q = self._inside(s_query)
+        # the slope and curvature from the stacked polynomial: bit-identical to derivatives()
+        out = self._get_spline()(q) if derivative == 0 else self._get_stack()(q)[..., derivative]
         return float(out) if out.ndim == 0 else out
 
     def derivatives(self, s_query) -> tuple:
@@ -233,9 +249,32 @@ class Profile:
             ``(z, dz/ds, d2z/ds2)`` [m, m/m, 1/m], each shaped like ``s_query``
             and equal to :meth:`at` with ``derivative=0, 1, 2``.
         """
+        out = self._get_stack()(self._inside(s_query))
+        return out[..., 0], out[..., 1], out[..., 2]
+
+    def channels(self, s_query, speed) -> np.ndarray:
+        """Track input channels ``(z, v dz/ds, v^2 d2z/ds2)`` at speed ``v`` (Eq. 5-2a-c).
+
+        The irregularity, its time rate and its time acceleration seen by a
+        wheelset passing ``s_query`` at constant speed (``d/dt = v d/ds``), from one
+        interval search per point.
+
+        Parameters
+        ----------
+        s_query : array_like
+            Positions inside ``[s[0], s[-1]]``, as for :meth:`at`. [m]
+        speed : float
+            Speed, > 0. [m/s]
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape ``s_query.shape + (3,)``: [m], [m/s], [m/s^2].
+        """
         q = self._inside(s_query)
-        spline = self._get_spline()
-        return tuple(np.asarray(spline(q, nu=k)) for k in range(3))
+        stack = self._get_stack()
+        v = check_positive("speed", speed)
+        return PPoly.construct_fast(stack.c * np.array([1.0, v, v * v]), stack.x)(q)
 
     def _inside(self, s_query) -> np.ndarray:
         """``s_query`` as finite floats inside the profile (clipped to its ends)."""

@@ -134,11 +134,10 @@ def track_inputs(vehicle, profile, speed, t, s0):
     a = vehicle.wheelset_distances
     n_w = a.size
     pos = s0 + speed * t[None, :] - a[:, None]
-    z = profile.derivatives(pos)
+    z = profile.channels(pos, speed)  # (n_w, N, 3): zt, zt_dot, zt_ddot per wheelset
     U = np.empty((3 * n_w, t.size))
-    U[0 : 2 * n_w : 2] = z[0]
-    np.multiply(z[1], speed, out=U[1 : 2 * n_w : 2])
-    np.multiply(z[2], speed**2, out=U[2 * n_w :])
+    U[: 2 * n_w].reshape(n_w, 2, t.size)[...] = z[:, :, :2].transpose(0, 2, 1)
+    U[2 * n_w :] = z[:, :, 2]
     return U
 
 
