@@ -337,13 +337,13 @@ def check_frequency_array(
         raise ParameterError(name, values, "must be an array of real numbers") from None
     if arr.ndim != 1 or arr.size == 0:
         raise ParameterError(name, values, "must be a non-empty 1-D array")
-    if not np.all(np.isfinite(arr)):
+    if not np.isfinite(arr).all():
         raise ParameterError(name, values, "must contain only finite numbers (no NaN or inf)")
     if allow_zero:
-        if np.any(arr < 0):
+        if (arr < 0).any():
             raise ParameterError(name, values, "must contain only values >= 0")
-    elif np.any(arr <= 0):
+    elif (arr <= 0).any():
         raise ParameterError(name, values, "must contain only values > 0")
-    if maximum is not None and np.any(arr > maximum):
+    if maximum is not None and (arr > maximum).any():
         raise ParameterError(name, float(arr.max()), f"must not exceed {maximum:g}")
     return arr

@@ -19,10 +19,9 @@ import numpy as np
 import pytest
 
 import railctl
+from railctl.analysis.frequency.channels import channel_weights, combine_wheelsets
 from railctl.analysis.frequency.frf import (
     FRF_METHODS,
-    channel_weights,
-    combine_wheelsets,
     default_output,
     find_peaks,
     frd,

@@ -14,7 +14,8 @@ import pytest
 from test_frf import RTOL, direct, mixed_modes, rel_err
 
 import railctl
-from railctl.analysis.frequency.frf import channel_weights, frf, track_channels
+from railctl.analysis.frequency.channels import channel_weights, track_channels
+from railctl.analysis.frequency.frf import frf
 from railctl.analysis.frequency.kernel import delay_weights, ss_frf, ss_frf_delayed
 from railctl.analysis.frequency.pairs import numerators, pair_sum, real_modes
 from railctl.errors import ParameterError
@@ -128,3 +129,16 @@ def test_delayed_kernel_validation():
     zero = np.zeros(6, dtype=int)
     H = ss_frf(A, B, C, D, W)
     assert rel_err(ss_frf_delayed(A, B, C, D, W, zero, zero), H.sum(axis=2)) < RTOL
+
+
+def test_frequency_order_does_not_matter():
+    # sorted frequencies split into regions by two searches, any other order by masks:
+    # both must give the same response (negative frequencies: the conjugate response)
+    A, B, C, D, delays, powers = delayed_system()
+    rng = np.random.default_rng(0)
+    perm = rng.permutation(W.size)
+    ref = ss_frf(A, B, C, D, W)
+    assert rel_err(ss_frf(A, B, C, D, W[perm]), ref[perm]) < 1e-13
+    assert rel_err(ss_frf(A, B, C, D, -W[::-1]), ref[::-1].conj()) < 1e-13
+    Y = ss_frf_delayed(A, B, C, D, W, delays, powers)
+    assert rel_err(ss_frf_delayed(A, B, C, D, W[perm], delays, powers), Y[perm]) < 1e-13

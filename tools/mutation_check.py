@@ -78,8 +78,8 @@ MUTATIONS = [
     (
         "track derivative channels: the numerator's shift by the channel's power",
         "railctl/analysis/frequency/pairs.py",
-        "cp[k + 1, :, g] += modes.alpha[:, i]",
-        "cp[k, :, g] += modes.alpha[:, i]",
+        "take[1, powers + 1, groups, i] = 1.0",
+        "take[1, powers, groups, i] = 1.0",
         ["tests/test_frf.py", "tests/test_frf_pairs.py"],
     ),
     (

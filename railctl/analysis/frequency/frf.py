@@ -19,10 +19,13 @@ Hessenberg fallback) lives in :mod:`railctl.analysis.frequency.kernel`.
 
 from __future__ import annotations
 
+import weakref
+
 import control
 import numpy as np
 
-from railctl.analysis.frequency.kernel import delay_weights, ss_frf, ss_frf_delayed
+from railctl.analysis.frequency.channels import combine_wheelsets, track_channels
+from railctl.analysis.frequency.kernel import ss_frf, ss_frf_delayed
 from railctl.analysis.modal.modes import modes
 from railctl.analysis.system import as_track_system, signal_view
 from railctl.config import public_entry
@@ -32,14 +35,10 @@ from railctl.errors import (
     check_choice,
     check_frequency_array,
     check_names,
-    check_positive,
     check_speed,
 )
 
 __all__ = [
-    "channel_weights",
-    "track_channels",
-    "combine_wheelsets",
     "frf",
     "frf_matrix",
     "frd",
@@ -120,86 +119,6 @@ def _check_speed(vehicle, speed):
     return check_speed("speed", speed)
 
 
-def channel_weights(omega, distances, speed, n_wheelsets) -> np.ndarray:
-    """Weights of the track input channels per unit irregularity (Eq. 5-2a-c).
-
-    Parameters
-    ----------
-    omega : array_like
-        Circular frequencies. [rad/s]
-    distances : array_like, shape (n_wheelsets,)
-        Distance ``a_i`` of each wheelset behind the leading one. [m]
-    speed : float or None
-        Vehicle speed; may be None only if every ``a_i`` is 0. [m/s]
-    n_wheelsets : int
-
-    Returns
-    -------
-    ndarray of complex, shape (n_omega, 3 n_wheelsets)
-        In the input order ``zt1, zt1_dot, ..., ztN_dot, zt1_ddot, ..., ztN_ddot``:
-        ``exp(-i w a_i / v) * (1, i w, (i w)^2)``.
-    """
-    w = np.asarray(omega, dtype=float).reshape(-1)
-    return delay_weights(*track_channels(distances, speed, n_wheelsets), w).T
-
-
-def track_channels(distances, speed, n_wheelsets):
-    """Delay and derivative order of each track input channel (Eq. 5-2a-c).
-
-    Parameters
-    ----------
-    distances, speed, n_wheelsets
-        As for :func:`channel_weights`.
-
-    Returns
-    -------
-    delays : ndarray, shape (3 n_wheelsets,)
-        ``a_i / v`` of the channel's wheelset. [s]
-    powers : ndarray of int, shape (3 n_wheelsets,)
-        0, 1, 2 for ``zt_i``, ``zt_i_dot``, ``zt_i_ddot``; input order as
-        :func:`channel_weights`.
-    """
-    a = np.asarray(distances, dtype=float).reshape(-1)
-    if a.size != n_wheelsets:
-        raise ParameterError(
-            "distances", a.tolist(), f"must have {n_wheelsets} entries (one per wheelset)"
-        )
-    if speed is None and np.any(a != 0):
-        raise ParameterError("speed", None, "is required (> 0, m/s) when the wheelsets are apart")
-    tau = a / check_positive("speed", speed) if speed is not None else a
-    delays = np.concatenate([np.repeat(tau, 2), tau])
-    powers = np.concatenate([np.tile([0, 1], n_wheelsets), np.full(n_wheelsets, 2)])
-    return delays, powers
-
-
-def combine_wheelsets(H_raw, omega, distances, speed, n_wheelsets) -> np.ndarray:
-    """Response per unit irregularity from the per-channel FRF (Eq. 5-2b,c, exact delays).
-
-    ``H(w) = sum_i exp(-i w a_i / v) [H_zt_i + (i w) H_zt_i_dot + (i w)^2 H_zt_i_ddot]``
-
-    Parameters
-    ----------
-    H_raw : array_like of complex, shape (n_omega, n_out, 3 n_wheelsets)
-        FRF of the track channels, inputs in the order of ``VehicleModel.inputs``.
-    omega, distances, speed, n_wheelsets
-        As for :func:`channel_weights`.
-
-    Returns
-    -------
-    ndarray of complex, shape (n_omega, n_out)
-    """
-    H_raw = np.asarray(H_raw)
-    w = np.asarray(omega, dtype=float).reshape(-1)
-    if H_raw.ndim != 3 or H_raw.shape[0] != w.size or H_raw.shape[2] != 3 * n_wheelsets:
-        raise ParameterError(
-            "H_raw",
-            H_raw.shape,
-            f"must have shape (n_omega={w.size}, n_out, "
-            f"{3 * n_wheelsets}) (3 track channels per wheelset)",
-        )
-    return np.einsum("woi,wi->wo", H_raw, channel_weights(w, distances, speed, n_wheelsets))
-
-
 def _output_names(vehicle, output) -> list:
     names = list(check_names("output", output))
     for name in names:
@@ -239,12 +158,23 @@ def _derivative_source(vehicle, name, i, abcd):
     return i, 0
 
 
+_PLANS = weakref.WeakKeyDictionary()  # system -> {names: plan}; systems are read-only
+
+
 def _output_plan(vehicle, names):
-    """Unique source rows, index of each name into them, and the power of i w."""
-    abcd = vehicle.abcd()
-    pairs = [_derivative_source(vehicle, n, vehicle.output_row(n), abcd) for n in names]
-    rows, inverse = np.unique([p[0] for p in pairs], return_inverse=True)
-    return rows, inverse.reshape(-1), np.array([p[1] for p in pairs])
+    """Unique source rows, index of each name into them, and the power of i w
+    (read-only arrays, computed once per system and list of names)."""
+    plans = _PLANS.setdefault(vehicle, {})
+    key = tuple(names)
+    if key not in plans:
+        abcd = vehicle.abcd()
+        pairs = [_derivative_source(vehicle, n, vehicle.output_row(n), abcd) for n in names]
+        rows, inverse = np.unique([p[0] for p in pairs], return_inverse=True)
+        plan = (rows, inverse.reshape(-1), np.array([p[1] for p in pairs]))
+        for arr in plan:
+            arr.setflags(write=False)
+        plans[key] = plan
+    return plans[key]
 
 
 def _raw_control(vehicle, rows, cols, omega):
@@ -329,7 +259,7 @@ def frf(
     w = omega_from(f, omega)
     speed = _check_speed(vehicle, speed)
     names = _output_names(vehicle, output)
-    if per != "displacement" and np.any(w == 0):
+    if per != "displacement" and (w == 0).any():
         raise ParameterError(
             "f",
             0.0,
@@ -352,14 +282,30 @@ def frf(
             *track_channels(*args),
             method="auto" if method == "fast" else method,
         )
-    H = _finite(H, w).T[inverse]  # (n_names, n_freq)
-    if np.any(power == 1):  # derivative outputs: (i w)^k times the displacement (Eq. 5-42b)
-        H[power == 1] *= 1j * w
-    if np.any(power == 2):
-        H[power == 2] *= -w * w
-    if per != "displacement":
-        H = H / (1j * w) ** PER.index(per)
+    src = _finite(H, w).T  # (n_rows, n_freq)
+    # derivative outputs: (i w)^k times the displacement (Eq. 5-42b), shifted by `per`
+    shift = PER.index(per)
+    factors = {k: _power_factor(w, k - shift) for k in set(power.tolist())}
+    H = np.empty((len(names), w.size), dtype=complex)
+    for i, (r, k) in enumerate(zip(inverse, power)):
+        f = factors[k]
+        if f is None:
+            H[i] = src[r]
+        else:
+            np.multiply(src[r], f, out=H[i])
     return H[0] if isinstance(output, str) else H.T
+
+
+def _power_factor(w, k):
+    """``(i w)^k`` for k = -2..2 (None for 0), without complex powers: ``-w^2`` and
+    ``-1 / w^2`` real, ``i w`` and ``1 / (i w) = -i / w`` purely imaginary."""
+    if k == 0:
+        return None
+    if k == 1:
+        return 1j * w
+    if k == 2:
+        return -w * w
+    return -1j / w if k == -1 else -1.0 / (w * w)
 
 
 @public_entry

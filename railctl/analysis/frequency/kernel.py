@@ -83,7 +83,7 @@ def _system_arrays(A, B, C, D):
     if D.shape != (C.shape[0], B.shape[1]):
         raise ParameterError("D", D.shape, f"must have shape {(C.shape[0], B.shape[1])}")
     for name, x in zip("ABCD", (A, B, C, D)):
-        if not np.all(np.isfinite(x)):
+        if not np.isfinite(x).all():
             raise ParameterError(name, "non-finite entries", "must contain finite numbers only")
     return A, B, C, D
 
@@ -97,7 +97,7 @@ def _balance(A, B, C):
 def _eig(Ab):
     lam, V = np.linalg.eig(Ab)
     with np.errstate(all="ignore"):
-        kappa = float(np.linalg.cond(V)) if np.all(np.isfinite(V)) else np.inf
+        kappa = float(np.linalg.cond(V)) if np.isfinite(V).all() else np.inf
     return lam, V, (kappa if np.isfinite(kappa) else np.inf)
 
 
@@ -165,10 +165,17 @@ def _regions(lam, w):
     modes give only the remainder of the Taylor / Laurent series of
     ``1 / (s - lambda)`` (see :func:`_remainder`). Contiguous groups are slices.
     """
-    mag, wa = np.abs(lam), np.abs(w)
+    mag = np.abs(lam)
     nonsingular = mag.min() > 1e-12 * mag.max()
-    lo = (wa <= _SERIES_RATIO * mag.min()) if nonsingular else np.zeros(w.size, bool)
-    hi = (wa >= mag.max() / _SERIES_RATIO) & ~lo
+    t_lo, t_hi = (_SERIES_RATIO * mag.min() if nonsingular else -1.0), mag.max() / _SERIES_RATIO
+    if w.size and w[0] >= 0.0 and np.all(w[1:] >= w[:-1]):  # sorted, >= 0: two searches
+        i_lo = int(np.searchsorted(w, t_lo, side="right"))
+        i_hi = max(i_lo, int(np.searchsorted(w, t_hi, side="left")))
+        parts = ((i_lo, i_hi, "plain"), (0, i_lo, "zero"), (i_hi, w.size, "inf"))
+        return [(slice(a, b), kind) for a, b, kind in parts if b > a]
+    wa = np.abs(w)
+    lo = wa <= t_lo
+    hi = (wa >= t_hi) & ~lo
     out = []
     for mask, kind in ((~(lo | hi), "plain"), (lo, "zero"), (hi, "inf")):
         where = np.flatnonzero(mask)
@@ -268,13 +275,20 @@ def _track_weights(track, w):
     return delay_weights(track[0], track[1], w)
 
 
-def _modal_frf(Ab, Bb, Cb, D, s, weights=None, eig=None, track=None):
+def _residues(lam, W, U, n_out, n_in, live):
+    """Complex residues of every channel, (n_out n_in, n)."""
+    PT = np.zeros((n_out, n_in, lam.size), dtype=complex)
+    PT[:, live] = W[:, None, :] * U.T[None, :, :]
+    return PT.reshape(n_out * n_in, lam.size)
+
+
+def _modal_frf(Ab, Bb, Cb, D, w, weights=None, eig=None, track=None):
     """Modal kernel with direct series terms at both ends (see module docstring).
 
-    Frequencies in blocks of bounded memory. Without ``weights`` or ``track``:
-    shape (m, n_out, n_in). With ``weights`` of shape (n_in, m), or ``track =
-    (delays, powers)`` (weights ``exp(-i w delays_i) (i w)^powers_i``): the
-    weighted sum over the inputs, shape (m, n_out). For a real system the
+    Frequencies ``w`` [rad/s] in blocks of bounded memory. Without ``weights``
+    or ``track``: shape (m, n_out, n_in). With ``weights`` of shape (n_in, m), or
+    ``track = (delays, powers)`` (weights ``exp(-i w delays_i) (i w)^powers_i``):
+    the weighted sum over the inputs, shape (m, n_out). For a real system the
     plain region is summed in real form (:mod:`.pairs`), a track-weighted one
     with the channels of equal delay combined into one numerator.
     """
@@ -283,13 +297,7 @@ def _modal_frf(Ab, Bb, Cb, D, s, weights=None, eig=None, track=None):
     live = np.flatnonzero(np.any(Bb != 0, axis=0))  # inputs that drive the states
     W, U = Cb @ V, np.linalg.solve(V, Bb[:, live])
     weighted = weights is not None or track is not None
-    PT = None
-    if not weighted:
-        PT = np.zeros((n_out, n_in, lam.size), dtype=complex)
-        PT[:, live] = W[:, None, :] * U.T[None, :, :]  # residues
-        PT = PT.reshape(n_out * n_in, lam.size)
     step = max(64, _CHUNK_BYTES // (16 * (lam.size + 2 * n_out * n_in)))  # bounded memory
-    modal = (lam, W, U, PT, live)
     real = np.isrealobj(Ab) and np.isrealobj(Bb) and np.isrealobj(Cb)  # residue pairs conjugate
     modes = real_modes(lam, W, U, n_in, live) if real else None
     fused = None
@@ -298,35 +306,39 @@ def _modal_frf(Ab, Bb, Cb, D, s, weights=None, eig=None, track=None):
         fused = numerators(modes, D, track[1], group.reshape(-1)) + (delays,)
     elif modes is not None:
         fused = numerators(modes, D) + (None,)
-    H = np.empty((n_out * (1 if weighted else n_in), s.size), dtype=complex)
+    H = np.empty((n_out * (1 if weighted else n_in), w.size), dtype=complex)
+    modal = None
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for idx, kind in _regions(lam, s.imag):
+        for idx, kind in _regions(lam, w):
             if kind == "plain" and fused is not None and weights is None:
                 if isinstance(idx, slice):  # written in place, no second copy
-                    pair_sum(modes, *fused[:3], s[idx].imag, fused[3], out=H[:, idx])
+                    pair_sum(modes, *fused[:3], w[idx], fused[3], out=H[:, idx])
                 else:
-                    H[:, idx] = pair_sum(modes, *fused[:3], s[idx].imag, fused[3])
+                    H[:, idx] = pair_sum(modes, *fused[:3], w[idx], fused[3])
                 continue
+            if modal is None:
+                PT = None if weighted else _residues(lam, W, U, n_out, n_in, live)
+                modal = (lam, W, U, PT, live)
             M = (
                 np.asarray(D, dtype=complex)[None]
                 if kind == "plain"
                 else _series(Ab, Bb, Cb, D, MOMENT_TERMS, kind == "zero")
             )
-            pos = np.arange(s.size)[idx]
+            pos = np.arange(w.size)[idx]
             for a in range(0, pos.size, step):
                 sel = pos[a : a + step]
                 sel = sel if isinstance(idx, np.ndarray) else slice(sel[0], sel[-1] + 1)
                 c = weights[:, sel] if weights is not None else None
-                c = _track_weights(track, s[sel].imag) if track is not None else c
+                c = _track_weights(track, w[sel]) if track is not None else c
                 if kind == "plain" and fused is not None:  # general weights, real form
-                    Hp = pair_sum(modes, *fused[:3], s[sel].imag)
+                    Hp = pair_sum(modes, *fused[:3], w[sel])
                     H[:, sel] = np.einsum("oim,im->om", Hp.reshape(n_out, n_in, -1), c)
                     continue
                 H[:, sel] = _modal_group(
-                    modal, M, s[sel], kind, c, None if c is None else _mm(U, c[live])
+                    modal, M, 1j * w[sel], kind, c, None if c is None else _mm(U, c[live])
                 )
     shape = (n_out,) if weighted else (n_out, n_in)
-    return np.moveaxis(H.reshape(shape + (s.size,)), -1, 0)
+    return np.moveaxis(H.reshape(shape + (w.size,)), -1, 0)
 
 
 def _hessenberg_solve(Hh, Bq, s):
@@ -382,7 +394,7 @@ def _omega_array(omega) -> np.ndarray:
         w = np.atleast_1d(np.asarray(omega, dtype=float))
     except (TypeError, ValueError):
         raise ParameterError("omega", omega, "must be an array of real numbers") from None
-    if w.ndim != 1 or not np.all(np.isfinite(w)):
+    if w.ndim != 1 or not np.isfinite(w).all():
         raise ParameterError("omega", omega, "must be a 1-D array of finite numbers")
     return w
 
@@ -390,12 +402,12 @@ def _omega_array(omega) -> np.ndarray:
 def _check_track(delays, powers, n_in):
     """``(delays, powers)`` as float and int arrays of one entry per input, or an error."""
     d = np.asarray(delays, dtype=float).reshape(-1)
-    if d.size != n_in or not np.all(np.isfinite(d)):
+    if d.size != n_in or not np.isfinite(d).all():
         raise ParameterError(
             "delays", d.tolist(), f"must be {n_in} finite numbers [s] (one per input)"
         )
     k = np.asarray(powers).reshape(-1)
-    if k.size != n_in or k.dtype.kind not in "iu" or np.any(k < 0):
+    if k.size != n_in or k.dtype.kind not in "iu" or (k < 0).any():
         raise ParameterError("powers", k.tolist(), f"must be {n_in} integers >= 0 (one per input)")
     return d, k.astype(int)
 
@@ -403,34 +415,34 @@ def _check_track(delays, powers, n_in):
 def _kernel(A, B, C, D, omega, weights, method, track=None):
     check_choice("method", method, KERNEL_METHODS)
     A, B, C, D = _system_arrays(A, B, C, D)
-    s = 1j * _omega_array(omega)
+    w = _omega_array(omega)
     if weights is not None:
         weights = np.asarray(weights, dtype=complex)
-        if weights.shape != (s.size, B.shape[1]) or not np.all(np.isfinite(weights)):
+        if weights.shape != (w.size, B.shape[1]) or not np.isfinite(weights).all():
             raise ParameterError(
                 "weights",
                 weights.shape,
-                f"must be finite with shape (n_omega, n_in) = {(s.size, B.shape[1])}",
+                f"must be finite with shape (n_omega, n_in) = {(w.size, B.shape[1])}",
             )
     if track is not None:
         track = _check_track(*track, B.shape[1])
     if A.shape[0] == 0 or method == "hessenberg":
-        weights = _track_weights(track, s.imag).T if track is not None else weights
+        weights = _track_weights(track, w).T if track is not None else weights
     if A.shape[0] == 0:
         Dc = D.astype(complex)
         return (
             weights @ Dc.T
             if weights is not None
-            else np.broadcast_to(Dc, (s.size,) + D.shape).copy()
+            else np.broadcast_to(Dc, (w.size,) + D.shape).copy()
         )
     Ab, Bb, Cb = _balance(A, B, C)
     if method == "hessenberg":
-        return _hessenberg_frf(Ab, Bb, Cb, D, s, weights)
+        return _hessenberg_frf(Ab, Bb, Cb, D, 1j * w, weights)
     eig = _eig(Ab)
-    if method == "auto" and not (eig[2] <= MODAL_COND_LIMIT and np.all(np.isfinite(eig[0]))):
-        weights = _track_weights(track, s.imag).T if track is not None else weights
-        return _hessenberg_frf(Ab, Bb, Cb, D, s, weights)
-    return _modal_frf(Ab, Bb, Cb, D, s, None if weights is None else weights.T, eig, track)
+    if method == "auto" and not (eig[2] <= MODAL_COND_LIMIT and np.isfinite(eig[0]).all()):
+        weights = _track_weights(track, w).T if track is not None else weights
+        return _hessenberg_frf(Ab, Bb, Cb, D, 1j * w, weights)
+    return _modal_frf(Ab, Bb, Cb, D, w, None if weights is None else weights.T, eig, track)
 
 
 @public_entry

@@ -126,14 +126,16 @@ def numerators(modes, D, powers=None, groups=None):
         d[0] = D.reshape(-1)
         return cp, cr, d
     n_g, J = int(groups.max()) + 1, int(powers.max()) + 1
-    cp = np.zeros((J + 1, n_out, n_g, modes.M.size))
-    cr = np.zeros((J + 1, n_out, n_g, modes.ar.size))
-    d = np.zeros((J + 1, n_out, n_g))
-    for i, (k, g) in enumerate(zip(powers, groups)):
-        cp[k, :, g] += modes.beta[:, i]
-        cp[k + 1, :, g] += modes.alpha[:, i]
-        cr[k, :, g] += modes.rr[:, i]
-        d[k, :, g] += D[:, i]
+    # one-hot maps input i -> (power, group) and (power + 1, group): the sums over the
+    # inputs of a group as two products instead of a loop over the inputs
+    take = np.zeros((2, J + 1, n_g, n_in))
+    i = np.arange(n_in)
+    take[0, powers, groups, i] = 1.0
+    take[1, powers + 1, groups, i] = 1.0
+    cp = np.einsum("jgi,oip->jogp", take[0], modes.beta)
+    cp += np.einsum("jgi,oip->jogp", take[1], modes.alpha)
+    cr = np.einsum("jgi,oip->jogp", take[0], modes.rr)
+    d = np.einsum("jgi,oi->jog", take[0], D)
     E = n_out * n_g
     return cp.reshape(J + 1, E, -1), cr.reshape(J + 1, E, -1), d.reshape(J + 1, E)
 
