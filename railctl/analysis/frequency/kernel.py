@@ -11,8 +11,9 @@ Kernel methods (:func:`ss_frf`)
     (``D - C A^-1 B``, ``-C A^-2 B``, ...) or of the Laurent series at
     infinity (``D``, ``C B``, ``C A B``, ...) are evaluated directly and only the
     remainder comes from the modes. For a real A the conjugate pairs are
-    summed in real arithmetic (:func:`_pair_group`): half the modes, real
-    products, no complex division.
+    summed in real arithmetic (:mod:`railctl.analysis.frequency.pairs`): half
+    the modes, real products, no complex division; delayed derivative inputs
+    (:func:`ss_frf_delayed`) share one numerator per mode and delay.
 ``"hessenberg"``
     ``A = Q H Q^*`` once (:func:`scipy.linalg.hessenberg`), then the shifted
     Hessenberg systems ``(i w I - H) X = Q^* B`` are solved for all frequencies
