@@ -94,8 +94,10 @@ def omega_from(f, omega, *, allow_zero: bool = True) -> np.ndarray:
 def _finite(H, w):
     """``H`` if finite; at a pole on the frequency axis (0 Hz with a rigid-body mode,
     an undamped resonance) a :class:`ParameterError` naming the frequency."""
+    if np.isfinite(H).all():
+        return H
     bad = ~np.all(np.isfinite(H.reshape(H.shape[0], -1)), axis=1)
-    if np.any(bad):
+    if bad.any():
         raise ParameterError(
             "f",
             float(w[bad][0] / (2 * np.pi)),

@@ -89,9 +89,25 @@ def _system_arrays(A, B, C, D):
     return A, B, C, D
 
 
+_GEBAL = {
+    np.dtype(float): scipy.linalg.lapack.dgebal,
+    np.dtype(complex): scipy.linalg.lapack.zgebal,
+}
+
+
 def _balance(A, B, C):
-    """Exact diagonal similarity ``T^-1 A T`` (powers of two) and the matching B, C."""
-    Ab, (scale, _) = scipy.linalg.matrix_balance(A, permute=False, separate=True)
+    """Exact diagonal similarity ``T^-1 A T`` (powers of two) and the matching B, C.
+
+    LAPACK's ``gebal`` without permutations, called directly (what
+    :func:`scipy.linalg.matrix_balance` with ``permute=False`` calls, less its
+    wrapper: a tenth of the time on a small system)."""
+    gebal = _GEBAL.get(A.dtype)
+    if gebal is None:
+        Ab, (scale, _) = scipy.linalg.matrix_balance(A, permute=False, separate=True)
+    else:
+        Ab, _, _, scale, info = gebal(A, permute=0, scale=1)
+        if info != 0:  # pragma: no cover (gebal fails only on invalid arguments)
+            raise ParameterError("A", A.shape, "could not be balanced (LAPACK gebal)")
     return Ab, B / scale[:, None], C * scale[None, :]
 
 
