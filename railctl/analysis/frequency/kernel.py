@@ -89,6 +89,7 @@ def _system_arrays(A, B, C, D):
     return A, B, C, D
 
 
+_DGEEV, _ZGESDD = scipy.linalg.lapack.dgeev, scipy.linalg.lapack.zgesdd
 _GEBAL = {
     np.dtype(float): scipy.linalg.lapack.dgebal,
     np.dtype(complex): scipy.linalg.lapack.zgebal,
@@ -112,9 +113,26 @@ def _balance(A, B, C):
 
 
 def _eig(Ab):
-    lam, V = np.linalg.eig(Ab)
+    """Eigenvalues, eigenvectors and ``cond(V)`` (2-norm) of the balanced matrix.
+
+    A real matrix goes to LAPACK's ``dgeev`` and ``zgesdd`` directly (numpy's
+    wrappers cost more than the routines on a small system); the eigenvectors
+    of a conjugate pair are ``vr[:, j] +/- i vr[:, j+1]``, as numpy builds them."""
+    lam = V = None
+    if Ab.dtype == np.float64 and Ab.size:
+        wr, wi, _, vr, info = _DGEEV(Ab, compute_vl=0)
+        if info == 0:
+            lam, V = wr + 1j * wi, vr.astype(complex)
+            up = np.flatnonzero(wi > 0)
+            V[:, up] += 1j * vr[:, up + 1]
+            V[:, up + 1] = V[:, up].conj()
+    if lam is None:
+        lam, V = np.linalg.eig(Ab)
+    if not np.isfinite(V).all():
+        return lam, V, np.inf
+    sv, info = _ZGESDD(V, compute_uv=0)[1::2]
     with np.errstate(all="ignore"):
-        kappa = float(np.linalg.cond(V)) if np.isfinite(V).all() else np.inf
+        kappa = float(sv[0] / sv[-1]) if info == 0 else float(np.linalg.cond(V))
     return lam, V, (kappa if np.isfinite(kappa) else np.inf)
 
 
