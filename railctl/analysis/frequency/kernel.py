@@ -39,10 +39,9 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg
 
+from railctl.analysis.frequency.pairs import numerators, pair_sum, real_modes
 from railctl.config import public_entry
 from railctl.errors import ParameterError, check_choice
-
-from .pairs import numerators, pair_sum, real_modes
 
 __all__ = [
     "ss_frf",
@@ -296,6 +295,7 @@ def delay_weights(delays, powers, omega) -> np.ndarray:
     ndarray of complex, shape (n_in, m)
         ``(i w)^k`` by repeated products, so ``(i w)^2 = -w^2`` exactly.
     """
+    delays, powers, omega = np.asarray(delays, float), np.asarray(powers), np.asarray(omega, float)
     taus, which = np.unique(delays, return_inverse=True)
     phase = taus[:, None] * omega  # trigonometry once per distinct delay
     out = (np.cos(phase) - 1j * np.sin(phase))[which.reshape(-1)]
@@ -304,10 +304,6 @@ def delay_weights(delays, powers, omega) -> np.ndarray:
         s_k = s_k * (1j * omega)
         out[powers == k] *= s_k
     return out
-
-
-def _track_weights(track, w):
-    return delay_weights(track[0], track[1], w)
 
 
 def _residues(lam, W, U, n_out, n_in, live):
@@ -364,7 +360,7 @@ def _modal_frf(Ab, Bb, Cb, D, w, weights=None, eig=None, track=None):
                 sel = pos[a : a + step]
                 sel = sel if isinstance(idx, np.ndarray) else slice(sel[0], sel[-1] + 1)
                 c = weights[:, sel] if weights is not None else None
-                c = _track_weights(track, w[sel]) if track is not None else c
+                c = delay_weights(*track, w[sel]) if track is not None else c
                 if kind == "plain" and fused is not None:  # general weights, real form
                     Hp = pair_sum(modes, *fused[:3], w[sel])
                     H[:, sel] = np.einsum("oim,im->om", Hp.reshape(n_out, n_in, -1), c)
@@ -462,7 +458,7 @@ def _kernel(A, B, C, D, omega, weights, method, track=None):
     if track is not None:
         track = _check_track(*track, B.shape[1])
     if A.shape[0] == 0 or method == "hessenberg":
-        weights = _track_weights(track, w).T if track is not None else weights
+        weights = delay_weights(*track, w).T if track is not None else weights
     if A.shape[0] == 0:
         Dc = D.astype(complex)
         return (
@@ -475,7 +471,7 @@ def _kernel(A, B, C, D, omega, weights, method, track=None):
         return _hessenberg_frf(Ab, Bb, Cb, D, 1j * w, weights)
     eig = _eig(Ab)
     if method == "auto" and not (eig[2] <= MODAL_COND_LIMIT and np.isfinite(eig[0]).all()):
-        weights = _track_weights(track, w).T if track is not None else weights
+        weights = delay_weights(*track, w).T if track is not None else weights
         return _hessenberg_frf(Ab, Bb, Cb, D, 1j * w, weights)
     return _modal_frf(Ab, Bb, Cb, D, w, None if weights is None else weights.T, eig, track)
 

@@ -171,14 +171,17 @@ def _assemble(Za, Zb, ja, jb, w, negw2, out_re, out_im):
         acc = Z[js[-1]]
         for j in range(js[-1] - 2, parity - 1, -2):
             acc *= negw2
-            if j in Z and (j > parity or parity):
-                acc += Z[j]
-            elif j in Z:  # the last step, written straight into the result
-                np.add(acc, Z[j], out=out)
+            if j not in Z:
+                continue
+            if j == 0:  # the last step of Re H, written straight into the result
+                np.add(acc, Z[0], out=out)
                 acc = None
                 break
-        if acc is not None:
-            np.multiply(acc, w, out=out) if parity else np.copyto(out, acc)
+            acc += Z[j]
+        if acc is not None and parity:
+            np.multiply(acc, w, out=out)
+        elif acc is not None:
+            np.copyto(out, acc)
 
 
 def pair_sum(modes, cp, cr, d, w, delays=None, out=None):
