@@ -314,6 +314,45 @@ def test_blas_guard_limits_and_restores():
         cfg.set_blas_threads(0)
 
 
+# Functions of railctl's public namespace that build or convert models and do no
+# linear algebra worth a guard; every other one is an analysis entry point.
+BUILDERS = {
+    "assemble",
+    "one_dof",
+    "two_dof",
+    "bounce_pitch",
+    "full_vehicle",
+    "train",
+    "load_vehicle",
+    "as_track_system",
+    "statistical_maximum",
+    "weighting",
+    "closed_loop",
+    "design_plant",
+}
+
+
+def test_every_analysis_entry_point_has_the_blas_guard():
+    # one guard (config.public_entry) at every public analysis, the lateral
+    # stability and the active-suspension design functions included
+    import railctl.active as active
+    import railctl.lateral as lateral
+
+    entries = [
+        (n, getattr(railctl, n))
+        for n in railctl.__all__
+        if callable(getattr(railctl, n))
+        and not isinstance(getattr(railctl, n), type)
+        and n not in BUILDERS
+    ]
+    entries += [
+        (n, getattr(lateral, n)) for n in ("speed_locus", "critical_speed", "critical_speed_map")
+    ]
+    entries += [(n, getattr(active, n)) for n in ("lqr_design", "comparison_table")]
+    missing = [n for n, f in entries if not hasattr(f, "__wrapped__")]
+    assert len(entries) >= 19 and missing == []
+
+
 @pytest.mark.parametrize(
     "track_input, per", [("displacement", "displacement"), ("velocity", "velocity")]
 )

@@ -22,6 +22,7 @@ import numpy as np
 from railctl.active.controllers import cascade
 from railctl.active.signals import as_controller, check_vehicle, unique_states
 from railctl.analysis.system import TRACK_RE
+from railctl.config import public_entry
 from railctl.errors import ParameterError
 
 __all__ = ["closed_loop", "loop_poles"]
@@ -184,6 +185,7 @@ def _feedback(vehicle, K, in_cols, out_rows):
     return A, B, C, D
 
 
+@public_entry
 def loop_poles(loop) -> np.ndarray:
     """Eigenvalues of a loop's A matrix. [1/s]"""
     return np.linalg.eigvals(np.asarray(loop.A, float))

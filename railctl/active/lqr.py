@@ -16,6 +16,7 @@ import control
 import numpy as np
 
 from railctl.active.plant import DesignPlant, synthesis
+from railctl.config import public_entry
 from railctl.errors import ParameterError
 
 __all__ = ["LQRDesign", "lqr_design"]
@@ -51,6 +52,7 @@ class LQRDesign:
     poles: np.ndarray
 
 
+@public_entry
 def lqr_design(plant: DesignPlant) -> LQRDesign:
     """LQR on the performance channels of a design plant (:func:`control.lqr`).
 

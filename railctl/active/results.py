@@ -33,6 +33,7 @@ from railctl.analysis.case import make_case
 from railctl.analysis.random.variance import rms
 from railctl.analysis.ride.comfort import comfort
 from railctl.analysis.system import as_track_system
+from railctl.config import public_entry
 from railctl.errors import ParameterError, RailctlError, check_positive
 
 __all__ = [
@@ -300,6 +301,7 @@ def strategy_systems(vehicle, track, speed, strategies=STRATEGIES, *, c_sky=None
     return out
 
 
+@public_entry
 def comparison_table(
     vehicle, track, speed, strategies=STRATEGIES, *, c_sky=None, output=None, systems=None
 ):
@@ -339,6 +341,7 @@ def comparison_table(
     )
 
 
+@public_entry
 def implementation_table(
     vehicle,
     track,

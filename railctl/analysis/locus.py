@@ -25,6 +25,7 @@ import control
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from railctl.config import public_entry
 from railctl.errors import ParameterError
 
 __all__ = ["track_branches", "PoleLocus", "pole_locus", "displacement_states"]
@@ -288,6 +289,7 @@ def _shapes(vectors, disp):
     return part / peak
 
 
+@public_entry
 def pole_locus(system_or_factory, parameter: str, values, *, ss_kwargs=None) -> PoleLocus:
     """Eigenvalues of a system over a parameter, tracked into continuous branches.
 

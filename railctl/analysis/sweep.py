@@ -45,7 +45,7 @@ from railctl.analysis.sweep_plan import (
     result_names,
     track_list,
 )
-from railctl.config import single_thread_blas
+from railctl.config import public_entry, single_thread_blas
 from railctl.errors import ParameterError
 
 __all__ = ["sweep", "rms_vs_speed"]
@@ -225,6 +225,7 @@ def _frame(plan: Plan, points: Points, several: bool, values, errors):
     return frame
 
 
+@public_entry
 def sweep(
     vehicle,
     speeds,
@@ -333,6 +334,7 @@ def sweep(
     return _frame(plan, points, several, values, messages)
 
 
+@public_entry
 def rms_vs_speed(
     vehicle,
     track,

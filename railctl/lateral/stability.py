@@ -20,6 +20,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from railctl.analysis.locus import PoleLocus, pole_locus
+from railctl.config import public_entry
 from railctl.errors import ParameterError, check_positive
 
 __all__ = [
@@ -105,6 +106,7 @@ def _speeds(name, speeds):
     return arr
 
 
+@public_entry
 def speed_locus(model, speeds) -> SpeedLocus:
     """Eigenvalues of a lateral model over speed, tracked into continuous branches.
 
@@ -233,6 +235,7 @@ def _mode_at(model, speed):
     return complex(lam[j]), {d: complex(c) for d, c in zip(model.dofs, part)}
 
 
+@public_entry
 def critical_speed(model, speeds=(1.0, 150.0), *, n=60) -> CriticalSpeed:
     """Lowest speed in a range at which the least-damped eigenvalue crosses zero.
 
@@ -278,6 +281,7 @@ def critical_speed(model, speeds=(1.0, 150.0), *, n=60) -> CriticalSpeed:
     return CriticalSpeed("critical", (lo, hi), float(vc), lam, shape)
 
 
+@public_entry
 def critical_speed_map(model, parameter: str, values, speeds=(1.0, 150.0), *, n=60):
     """Critical speed against one model parameter (e.g. conicity, kppsi, cspsi).
 

@@ -20,6 +20,7 @@ import numpy as np
 from railctl.analysis.ride.positions import position_outputs
 from railctl.analysis.sweep import sweep
 from railctl.analysis.system import signal_view
+from railctl.config import public_entry
 from railctl.errors import ParameterError, check_positive, lookup
 from railctl.track.spectra import get_track
 
@@ -328,6 +329,7 @@ class PositionMaps:
         return ax
 
 
+@public_entry
 def comfort_map(
     vehicle,
     tracks,

@@ -79,6 +79,7 @@ from railctl.analysis.simulation.sampling import TrackInputs
 from railctl.analysis.simulation.simulate import as_profile, quasi_static_state, time_grid
 from railctl.analysis.system import contact_output_names
 from railctl.analysis.validity import contact_loss_intervals
+from railctl.config import public_entry
 from railctl.errors import ParameterError, check_choice, check_positive
 
 __all__ = ["simulate_nonlinear", "CONTACT_MODELS", "SOLVER_METHODS"]
@@ -285,6 +286,7 @@ def _default_atol(model, atol):
     )
 
 
+@public_entry
 def simulate_nonlinear(
     vehicle,
     profile,
