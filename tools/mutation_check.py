@@ -78,8 +78,15 @@ MUTATIONS = [
     (
         "track derivative channels: the numerator's shift by the channel's power",
         "railctl/analysis/frequency/pairs.py",
-        "take[1, powers + 1, groups, i] = 1.0",
-        "take[1, powers, groups, i] = 1.0",
+        'cp += np.einsum("jgi,oip->jogp", take[shift + 1], modes.alpha)',
+        'cp += np.einsum("jgi,oip->jogp", take[shift], modes.alpha)',
+        ["tests/test_frf.py", "tests/test_frf_pairs.py"],
+    ),
+    (
+        "series regions in real form: the remainder's residue scaling at 0",
+        "railctl/analysis/frequency/kernel.py",
+        "scale = lam**-p if at_zero else lam**p",
+        "scale = lam**-(p - 1) if at_zero else lam**p",
         ["tests/test_frf.py", "tests/test_frf_pairs.py"],
     ),
     (

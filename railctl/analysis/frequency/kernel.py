@@ -313,6 +313,32 @@ def _residues(lam, W, U, n_out, n_in, live):
     return PT.reshape(n_out * n_in, lam.size)
 
 
+def _series_pairs(system, eig_parts, track, kind, w):
+    """A series region of a real system in real form (:func:`pair_sum`).
+
+    At 0 (``kind="zero"``): ``H = sum_(j<p) M_j s^j + s^p sum_k R_k lambda_k^-p / (s - lambda_k)``;
+    at infinity: ``s^p H = sum_(j<=p) M_j s^(p-j) + sum_k R_k lambda_k^p / (s - lambda_k)``
+    (``M_j`` of :func:`_series`, ``p`` = :data:`MOMENT_TERMS`): the remainder is a
+    modal sum with scaled residues, the series a polynomial of direct terms.
+    """
+    Ab, Bb, Cb, D = system
+    lam, W, U, live = eig_parts
+    p, at_zero = MOMENT_TERMS, kind == "zero"
+    M = _series(Ab, Bb, Cb, D, p, at_zero).real  # real for a real system
+    scale = lam**-p if at_zero else lam**p
+    modes = real_modes(lam, W, U * scale[:, None], Bb.shape[1], live)
+    poly, shift = (M, p) if at_zero else (M[::-1], 0)
+    if track is None:
+        Hs = pair_sum(modes, *numerators(modes, poly, shift=shift), w)
+    else:
+        delays, group = np.unique(track[0], return_inverse=True)
+        num = numerators(modes, poly, track[1], group.reshape(-1), shift=shift)
+        Hs = pair_sum(modes, *num, w, delays)
+    if not at_zero:
+        Hs *= (-1j) ** p / w**p  # s^-p = (i w)^-p
+    return Hs
+
+
 def _modal_frf(Ab, Bb, Cb, D, w, weights=None, eig=None, track=None):
     """Modal kernel with direct series terms at both ends (see module docstring).
 
@@ -346,6 +372,9 @@ def _modal_frf(Ab, Bb, Cb, D, w, weights=None, eig=None, track=None):
                     pair_sum(modes, *fused[:3], w[idx], fused[3], out=H[:, idx])
                 else:
                     H[:, idx] = pair_sum(modes, *fused[:3], w[idx], fused[3])
+                continue
+            if fused is not None and weights is None:  # a series region, in real form
+                H[:, idx] = _series_pairs((Ab, Bb, Cb, D), (lam, W, U, live), track, kind, w[idx])
                 continue
             if modal is None:
                 PT = None if weighted else _residues(lam, W, U, n_out, n_in, live)

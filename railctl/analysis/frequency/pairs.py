@@ -91,7 +91,7 @@ def real_modes(lam, W, U, n_in, live):
     return RealModes(a * a + b * b, a, lam[real].real, beta, alpha, rr)
 
 
-def numerators(modes, D, powers=None, groups=None):
+def numerators(modes, D, powers=None, groups=None, shift=0):
     """Numerator coefficients ``c_j`` per output, group and mode, and the direct terms.
 
     Without ``powers`` every channel is its own entry: ``c_0 = beta``,
@@ -99,13 +99,16 @@ def numerators(modes, D, powers=None, groups=None):
     ``powers`` (the power ``k_i`` of ``s`` weighting input ``i``) the inputs of
     each group (``groups[i]``, e.g. a wheelset) are summed as
     ``sum_i s^k_i H_i``: the numerators shift by ``k_i`` and ``D`` becomes a
-    polynomial too.
+    polynomial too. ``shift`` multiplies the modal part by ``s^shift`` (the
+    remainder of a series, :mod:`railctl.analysis.frequency.kernel`), and a
+    3-D ``D`` is a polynomial ``sum_j D[j] s^j`` of direct terms.
 
     Parameters
     ----------
     modes : RealModes
-    D : ndarray, shape (n_out, n_in)
+    D : ndarray, shape (n_out, n_in) or (q, n_out, n_in)
     powers, groups : ndarray of int, shape (n_in,), optional
+    shift : int
 
     Returns
     -------
@@ -116,26 +119,23 @@ def numerators(modes, D, powers=None, groups=None):
     d : ndarray, shape (J + 1, E)
         Direct-term polynomial.
     """
-    n_out, n_in = D.shape
+    Dp = D[None] if D.ndim == 2 else D
+    q, n_out, n_in = Dp.shape
     if powers is None:
-        shape = (2, n_out * n_in)
-        cp = np.stack([modes.beta, modes.alpha]).reshape(shape + (modes.M.size,))
-        cr = np.zeros(shape + (modes.ar.size,))
-        cr[0] = modes.rr.reshape(shape[1], -1)
-        d = np.zeros(shape)
-        d[0] = D.reshape(-1)
-        return cp, cr, d
-    n_g, J = int(groups.max()) + 1, int(powers.max()) + 1
-    # one-hot maps input i -> (power, group) and (power + 1, group): the sums over the
-    # inputs of a group as two products instead of a loop over the inputs
-    take = np.zeros((2, J + 1, n_g, n_in))
+        powers, groups = np.zeros(n_in, dtype=int), np.arange(n_in)
+    n_g = int(groups.max()) + 1
+    J = max(int(powers.max()) + shift + 1, int(powers.max()) + q - 1)
+    # one-hot maps input i -> (power, group): the sums over the inputs of a group
+    # as products instead of a loop over the inputs
+    take = np.zeros((J + 2, J + 1, n_g, n_in))  # take[t]: input i at power powers_i + t
     i = np.arange(n_in)
-    take[0, powers, groups, i] = 1.0
-    take[1, powers + 1, groups, i] = 1.0
-    cp = np.einsum("jgi,oip->jogp", take[0], modes.beta)
-    cp += np.einsum("jgi,oip->jogp", take[1], modes.alpha)
-    cr = np.einsum("jgi,oip->jogp", take[0], modes.rr)
-    d = np.einsum("jgi,oi->jog", take[0], D)
+    for t in range(min(J + 1, max(q, shift + 2))):
+        ok = powers + t <= J
+        take[t, (powers + t)[ok], groups[ok], i[ok]] = 1.0
+    cp = np.einsum("jgi,oip->jogp", take[shift], modes.beta)
+    cp += np.einsum("jgi,oip->jogp", take[shift + 1], modes.alpha)
+    cr = np.einsum("jgi,oip->jogp", take[shift], modes.rr)
+    d = sum(np.einsum("jgi,oi->jog", take[t], Dp[t]) for t in range(q))
     E = n_out * n_g
     return cp.reshape(J + 1, E, -1), cr.reshape(J + 1, E, -1), d.reshape(J + 1, E)
 
