@@ -8,7 +8,9 @@ numpy reference's time is the mean of ``NUMBER`` consecutive calls, as in a
 parameter study, python-control's a single call) and prints both times,
 their ratio and the largest relative difference of the two results, entry by
 entry. Targets: at least 100x ``control.frequency_response`` at >= 40
-states (difference <= 1e-9), and within 1.5x of a plain numpy modal sum in band
+states (difference <= 1e-9; with Slycot installed, as railctl requires,
+python-control evaluates through Slycot's ``tb05ad``; one information row
+times its pure-Python fallback instead), and within 1.5x of a plain numpy modal sum in band
 for the seed 2-DOF (the reference column is then the numpy modal sum: its
 eigen-decomposition, residues and one product over the frequencies).
 
@@ -124,6 +126,23 @@ def numpy_modal_sum(vehicle, output, w):
     return H[:, 0] + s * H[:, 1] + s * s * H[:, 2]
 
 
+def without_slycot(fn):
+    """``fn()`` with python-control's Slycot evaluation (``StateSpace.slycot_laub``,
+    Laub's method through ``tb05ad``) unavailable, so that its frequency response
+    takes the fallback it uses when Slycot is not installed (for reference: railctl
+    depends on Slycot, so the targets are measured against the Slycot route)."""
+    laub = control.StateSpace.slycot_laub
+
+    def missing(self, x):
+        raise ImportError("slycot hidden by the benchmark")
+
+    control.StateSpace.slycot_laub = missing
+    try:
+        return fn()
+    finally:
+        control.StateSpace.slycot_laub = laub
+
+
 def _row(label, fast, slow, repeat, target=None, bound=None, number_slow=1):
     # railctl's time: the mean of NUMBER consecutive calls (as in a parameter study);
     # a single call right after python-control's loop mostly measures the page faults
@@ -174,6 +193,16 @@ def main(argv=None):
             max(2, args.repeat // 3),
             "ratio >= 100",
             100,
+        )
+    )
+    rows.append(
+        _row(
+            "random stable 40 states vs control without slycot (its Python fallback)",
+            lambda: ss_frf(sys40.A, sys40.B, sys40.C, sys40.D, w),
+            lambda: without_slycot(
+                lambda: control.frequency_response(sys40, w).complex.transpose(2, 0, 1)
+            ),
+            2,
         )
     )
     cars, v = two_coupled_cars(), 200 / 3.6
