@@ -182,10 +182,10 @@ MUTATIONS = [
     ),
     (
         "simulation: track velocity without the speed",
-        "railctl/analysis/simulation/simulate.py",
-        "np.multiply(z[1], speed, out=U[1 : 2 * n_w : 2])",
-        "np.multiply(z[1], 1.0, out=U[1 : 2 * n_w : 2])",
-        ["tests/test_simulate.py"],
+        "railctl/track/profile.py",
+        "stack.c * np.array([1.0, v, v * v])",
+        "stack.c * np.array([1.0, 1.0, v * v])",
+        ["tests/test_simulate.py", "tests/test_track_profile.py"],
     ),
     (
         "nonlinear contact takes tension",
