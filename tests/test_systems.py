@@ -314,16 +314,9 @@ def test_blas_guard_limits_and_restores():
         cfg.set_blas_threads(0)
 
 
-# Functions of railctl's public namespace that build or convert models and do no
-# linear algebra worth a guard; every other one is an analysis entry point.
-BUILDERS = {
-    "assemble",
-    "one_dof",
-    "two_dof",
-    "bounce_pitch",
-    "full_vehicle",
-    "train",
-    "load_vehicle",
+# Public functions that build or convert systems and do no linear algebra worth a
+# guard, besides the model builders of railctl.models.
+NOT_ANALYSES = {
     "as_track_system",
     "statistical_maximum",
     "weighting",
@@ -339,11 +332,12 @@ def test_every_analysis_entry_point_has_the_blas_guard():
     import railctl.lateral as lateral
 
     entries = [
-        (n, getattr(railctl, n))
-        for n in railctl.__all__
-        if callable(getattr(railctl, n))
-        and not isinstance(getattr(railctl, n), type)
-        and n not in BUILDERS
+        (n, f)
+        for n, f in ((n, getattr(railctl, n)) for n in railctl.__all__)
+        if callable(f)
+        and not isinstance(f, type)
+        and not f.__module__.startswith("railctl.models")
+        and n not in NOT_ANALYSES
     ]
     entries += [
         (n, getattr(lateral, n)) for n in ("speed_locus", "critical_speed", "critical_speed_map")
