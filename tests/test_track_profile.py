@@ -61,6 +61,13 @@ def test_channels_are_the_time_derivatives_at_speed():
     np.testing.assert_array_equal(ch[..., 0], p.at(q))
     np.testing.assert_allclose(ch[..., 1], v * 1e-3 * (3 * q**2 - 4 * q + 1), rtol=1e-12)
     np.testing.assert_allclose(ch[..., 2], v * v * 1e-3 * (6 * q - 4), rtol=1e-12)
+    # positions over a few middle intervals only (the coefficients are sliced to them)
+    mid = np.array([2.3, 2.5, 2.6])
+    np.testing.assert_allclose(
+        p.channels(mid, v)[:, 1], v * 1e-3 * (3 * mid**2 - 4 * mid + 1), rtol=1e-12
+    )
+    np.testing.assert_array_equal(p.channels(mid, v)[:, 0], p.at(mid))
+    assert p.channels(np.zeros((0,)), v).shape == (0, 3)
     with pytest.raises(ParameterError, match="speed"):
         p.channels(q, 0.0)
     with pytest.raises(ParameterError, match=r"range \[0, 10\]"):

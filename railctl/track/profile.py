@@ -271,13 +271,24 @@ class Profile:
         numpy.ndarray
             Shape ``s_query.shape + (3,)``: [m], [m/s], [m/s^2].
         """
-        q = self._inside(s_query)
-        stack = self._get_stack()
         v = check_positive("speed", speed)
-        return PPoly.construct_fast(stack.c * np.array([1.0, v, v * v]), stack.x)(q)
+        q, span = self._inside_range(s_query)
+        stack = self._get_stack()
+        if span is None:
+            return np.zeros(q.shape + (3,))
+        # only the intervals the positions reach are scaled (a short run on a long profile)
+        x = stack.x
+        i0 = max(int(np.searchsorted(x, span[0], side="right")) - 1, 0)
+        i1 = min(int(np.searchsorted(x, span[1], side="right")) - 1, x.size - 2)
+        c = stack.c[:, i0 : i1 + 1] * np.array([1.0, v, v * v])
+        return PPoly.construct_fast(c, x[i0 : i1 + 2])(q)
 
     def _inside(self, s_query) -> np.ndarray:
         """``s_query`` as finite floats inside the profile (clipped to its ends)."""
+        return self._inside_range(s_query)[0]
+
+    def _inside_range(self, s_query):
+        """:meth:`_inside` and the clipped extremes of the positions (None if empty)."""
         try:
             if np.iscomplexobj(s_query):
                 raise TypeError("complex")
@@ -285,7 +296,7 @@ class Profile:
         except (TypeError, ValueError):
             raise ParameterError("s_query", s_query, "must be real numbers") from None
         if q.size == 0:
-            return q
+            return q, None
         q_lo, q_hi = float(q.min()), float(q.max())  # NaN and inf show in the extremes
         if not (math.isfinite(q_lo) and math.isfinite(q_hi)):
             raise ParameterError("s_query", s_query, "must be finite (no NaN or inf)")
@@ -295,7 +306,8 @@ class Profile:
             raise ParameterError(
                 "s_query", s_query, f"must lie inside the profile range [{lo:g}, {hi:g}] m"
             )
-        return np.clip(q, lo, hi) if q_lo < lo or q_hi > hi else q
+        span = (max(q_lo, lo), min(q_hi, hi))
+        return (np.clip(q, lo, hi) if q_lo < lo or q_hi > hi else q), span
 
     def to_csv(self, path) -> None:
         """Write the profile as CSV: a comment with the name, a header
