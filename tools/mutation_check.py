@@ -183,8 +183,8 @@ MUTATIONS = [
     (
         "simulation: track velocity without the speed",
         "railctl/track/profile.py",
-        "stack.c * np.array([1.0, v, v * v])",
-        "stack.c * np.array([1.0, 1.0, v * v])",
+        "c = stack.c[:, i0 : i1 + 1] * np.array([1.0, v, v * v])",
+        "c = stack.c[:, i0 : i1 + 1] * np.array([1.0, 1.0, v * v])",
         ["tests/test_simulate.py", "tests/test_track_profile.py"],
     ),
     (
