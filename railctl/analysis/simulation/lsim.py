@@ -366,6 +366,9 @@ def lsim_foh(
     x0 = np.zeros(n) if x0 is None else np.asarray(x0, dtype=float).reshape(n)
     used = np.flatnonzero(np.any(B != 0, axis=0) | np.any(D != 0, axis=0))
     B, D = B[:, used], D[:, used]  # drop inputs that act nowhere
+    # a contiguous run of used inputs is a view, not a copy of the whole input history
+    contiguous = used.size and used[-1] - used[0] + 1 == used.size
+    U_used = U[used[0] : used[-1] + 1] if contiguous else U[used]
     if return_x:
         C, D = np.vstack([C, np.eye(n)]), np.vstack([D, np.zeros((n, used.size))])
     basis = None if method == "blocked" else _modal_basis(A)
@@ -384,9 +387,9 @@ def lsim_foh(
             _watch_min(mins, Y, watch)
         elif basis is not None:
             plan = _ModalPlan(A, B, C, D, dt, basis)
-            Y = _modal_run(plan, U[used], x0, bar, watch, mins)
+            Y = _modal_run(plan, U_used, x0, bar, watch, mins)
         else:
-            Ut = np.ascontiguousarray(U[used].T)
+            Ut = np.ascontiguousarray(U_used.T)
             Y = _blocked_run(A, B, C, D, Ut, dt, x0, bar, watch, mins)
     finally:
         bar.close()
