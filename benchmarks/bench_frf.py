@@ -68,19 +68,7 @@ def random_stable(n=40, n_in=2, n_out=3, seed=20240611):
 def two_coupled_cars(k_contact=1.5e9):
     """Two full vehicles (Manchester benchmark values, as ``railctl.full_vehicle``)
     coupled at their ends, wheelsets on contact springs: 20 DOF, 40 states, 8 wheelsets."""
-    p = dict(
-        mc=32000.0,
-        Jc=1.97e6,
-        mb=2615.0,
-        Jb=1476.0,
-        mw=1813.0,
-        k1=2.4e6,
-        c1=8e3,
-        k2=0.86e6,
-        c2=40e3,
-        Lc=9.5,
-        Lb=1.28,
-    )
+    p = railctl.full_vehicle().params  # the Manchester values, from the one place they live
     bodies, wheelsets, elements = [], [], []
     for car in (1, 2):
         x0 = -25.0 * (car - 1)

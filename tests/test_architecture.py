@@ -16,6 +16,20 @@ import pytest
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 PKG = ROOT / "railctl"
 
+# The front ends (report, command line) may import every computing part.
+_FRONT = {
+    "errors",
+    "config",
+    "serialize",
+    "models",
+    "track",
+    "human",
+    "analysis",
+    "lateral",
+    "active",
+    "plot",
+    "railctl",
+}
 # Which top-level parts of railctl each part may import (docs/architecture.md, "Layers").
 ALLOWED = {
     "errors": set(),
@@ -28,33 +42,8 @@ ALLOWED = {
     "lateral": {"errors", "config", "analysis"},
     "active": {"errors", "config", "models", "track", "human", "analysis"},
     "plot": {"errors", "models", "track", "human", "analysis", "lateral", "active"},
-    "report": {
-        "errors",
-        "config",
-        "serialize",
-        "models",
-        "track",
-        "human",
-        "analysis",
-        "lateral",
-        "active",
-        "plot",
-        "railctl",
-    },
-    "cli": {
-        "errors",
-        "config",
-        "serialize",
-        "models",
-        "track",
-        "human",
-        "analysis",
-        "lateral",
-        "active",
-        "plot",
-        "report",
-        "railctl",
-    },
+    "report": _FRONT,
+    "cli": _FRONT | {"report"},
     "railctl": {"errors", "config", "models", "track", "human", "analysis", "lateral", "active"},
     "__main__": {"cli"},
 }

@@ -10,6 +10,8 @@ References:
   ~1e-5 (trapezoid on a 600-per-decade grid, Filon on the delay terms).
 """
 
+import dataclasses
+
 import control
 import numpy as np
 import pytest
@@ -20,7 +22,7 @@ import railctl
 from railctl.analysis.random import lagged
 from railctl.analysis.random.blocks import output_system, track_rows
 from railctl.analysis.random.covariance import stationary_covariance
-from railctl.analysis.system import TrackSystem, as_track_system
+from railctl.analysis.system import as_track_system
 from railctl.errors import InfiniteVarianceError, UnstableSystemError
 from railctl.track import seed_standard
 
@@ -70,26 +72,22 @@ def _reference_lagged(ts, track, speed, names, weightings=None):
     return var
 
 
+def _rescaled(ts, s):
+    """``ts`` in the state coordinates ``x' = x / s`` (exact for powers of two)."""
+    return dataclasses.replace(
+        ts,
+        A=ts.A * s[None, :] / s[:, None],
+        B=ts.B / s[:, None],
+        C=ts.C * s[None, :],
+        B_ext=ts.B_ext / s[:, None],
+    )
+
+
 def _balanced(ts):
     """The same system in exactly balanced coordinates (a power-of-two diagonal similarity:
     every result is mathematically unchanged, no rounding in the transformation)."""
     _, (s, _) = scipy.linalg.matrix_balance(ts.A, permute=False, separate=True)
-    return TrackSystem(
-        ts.A * s[None, :] / s[:, None],
-        ts.B / s[:, None],
-        ts.C * s[None, :],
-        ts.D,
-        ts.B_ext / s[:, None],
-        ts.D_ext,
-        ts.states,
-        ts.outputs,
-        ts.inputs,
-        ts.ext_inputs,
-        ts.wheelset_x,
-        ts.prefix,
-        ts.name,
-        ts.vehicle,
-    )
+    return _rescaled(ts, s)
 
 
 def coupled_cars(cars, k_c=1e6, c_c=2e4, spacing=25.0, end=12.5):
@@ -170,22 +168,7 @@ def test_invariant_under_exact_rescaling_of_the_states():
     # by 1.4e-7 under this same rescaling), so 1e-9 has a wide margin.
     ts = as_track_system(railctl.full_vehicle())
     s = 2.0 ** np.random.default_rng(1).integers(-6, 7, ts.nstates)
-    moved = TrackSystem(
-        ts.A * s[None, :] / s[:, None],
-        ts.B / s[:, None],
-        ts.C * s[None, :],
-        ts.D,
-        ts.B_ext,
-        ts.D_ext,
-        ts.states,
-        ts.outputs,
-        ts.inputs,
-        ts.ext_inputs,
-        ts.wheelset_x,
-        ts.prefix,
-        ts.name,
-        ts.vehicle,
-    )
+    moved = _rescaled(ts, s)
     outs = ["zc_ddot", "chic_ddot", "secondary1_defl"]
     a = lagged.lagged_variance(ts, TRK, 14.0, outs)
     b = lagged.lagged_variance(moved, TRK, 14.0, outs)
