@@ -313,13 +313,14 @@ def _residues(lam, W, U, n_out, n_in, live):
     return PT.reshape(n_out * n_in, lam.size)
 
 
-def _series_pairs(system, eig_parts, track, kind, w):
+def _series_pairs(system, eig_parts, grouping, kind, w):
     """A series region of a real system in real form (:func:`pair_sum`).
 
     At 0 (``kind="zero"``): ``H = sum_(j<p) M_j s^j + s^p sum_k R_k lambda_k^-p / (s - lambda_k)``;
     at infinity: ``s^p H = sum_(j<=p) M_j s^(p-j) + sum_k R_k lambda_k^p / (s - lambda_k)``
     (``M_j`` of :func:`_series`, ``p`` = :data:`MOMENT_TERMS`): the remainder is a
     modal sum with scaled residues, the series a polynomial of direct terms.
+    ``grouping`` is ``(powers, groups, delays)`` of delayed inputs, or None.
     """
     Ab, Bb, Cb, D = system
     lam, W, U, live = eig_parts
@@ -328,12 +329,11 @@ def _series_pairs(system, eig_parts, track, kind, w):
     scale = lam**-p if at_zero else lam**p
     modes = real_modes(lam, W, U * scale[:, None], Bb.shape[1], live)
     poly, shift = (M, p) if at_zero else (M[::-1], 0)
-    if track is None:
+    if grouping is None:
         Hs = pair_sum(modes, *numerators(modes, poly, shift=shift), w)
     else:
-        delays, group = np.unique(track[0], return_inverse=True)
-        num = numerators(modes, poly, track[1], group.reshape(-1), shift=shift)
-        Hs = pair_sum(modes, *num, w, delays)
+        powers, groups, delays = grouping
+        Hs = pair_sum(modes, *numerators(modes, poly, powers, groups, shift=shift), w, delays)
     if not at_zero:
         Hs *= (-1j) ** p / w**p  # s^-p = (i w)^-p
     return Hs
@@ -357,12 +357,12 @@ def _modal_frf(Ab, Bb, Cb, D, w, weights=None, eig=None, track=None):
     step = max(64, _CHUNK_BYTES // (16 * (lam.size + 2 * n_out * n_in)))  # bounded memory
     real = np.isrealobj(Ab) and np.isrealobj(Bb) and np.isrealobj(Cb)  # residue pairs conjugate
     modes = real_modes(lam, W, U, n_in, live) if real else None
-    fused = None
-    if modes is not None and track is not None:
+    grouping = None  # (powers, groups, delays): the inputs of equal delay form one group
+    if track is not None:
         delays, group = np.unique(track[0], return_inverse=True)
-        fused = numerators(modes, D, track[1], group.reshape(-1)) + (delays,)
-    elif modes is not None:
-        fused = numerators(modes, D) + (None,)
+        grouping = (track[1], group.reshape(-1), delays)
+    powers, groups, delays = grouping or (None, None, None)
+    fused = None if modes is None else numerators(modes, D, powers, groups) + (delays,)
     H = np.empty((n_out * (1 if weighted else n_in), w.size), dtype=complex)
     modal = None
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
@@ -374,7 +374,9 @@ def _modal_frf(Ab, Bb, Cb, D, w, weights=None, eig=None, track=None):
                     H[:, idx] = pair_sum(modes, *fused[:3], w[idx], fused[3])
                 continue
             if fused is not None and weights is None:  # a series region, in real form
-                H[:, idx] = _series_pairs((Ab, Bb, Cb, D), (lam, W, U, live), track, kind, w[idx])
+                H[:, idx] = _series_pairs(
+                    (Ab, Bb, Cb, D), (lam, W, U, live), grouping, kind, w[idx]
+                )
                 continue
             if modal is None:
                 PT = None if weighted else _residues(lam, W, U, n_out, n_in, live)
