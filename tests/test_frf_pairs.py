@@ -133,7 +133,8 @@ def test_delayed_kernel_validation():
 
 def test_frequency_order_does_not_matter():
     # sorted frequencies split into regions by two searches, any other order by masks:
-    # both must give the same response (negative frequencies: the conjugate response)
+    # both must give the same response (negative frequencies: the conjugate response).
+    # 1e-13: the same arithmetic per frequency, only the blocking differs (rounding)
     A, B, C, D, delays, powers = delayed_system()
     rng = np.random.default_rng(0)
     perm = rng.permutation(W.size)
